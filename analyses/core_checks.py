@@ -65,7 +65,7 @@ def model_rows():
                    f"({100 * (a_static / static - 1):+.2f} %)  min Re Z all {z_all:.3g} N s/m, "
                    f"seat pan {z_pan.real.min():.3g} at {f_band[z_pan.real.argmin()]:.2f} Hz  "
                    f"asym {sym:.1e}  |sys(jw)-resp| {gap:.1e}  "
-                   f"modal {ModalEvaluator(sys).modal}")
+                   f"modal channels {int(ModalEvaluator(sys).modal_channels.sum())}/{sys.noutputs * sys.ninputs}")
 
 
 def main() -> None:

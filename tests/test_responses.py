@@ -46,14 +46,36 @@ def test_stiff_lightly_damped_system_is_checked_and_solved():
 
 
 def test_model_responses_modal_equals_solve_pointwise(model):
+    """The response channels take the modal form and agree with the solve point by point;
+    every other channel agrees too, by whichever path its own check chose."""
     ev = ModalEvaluator(model.statespace())
-    assert ev.modal
     f = np.logspace(-1.5, 2, 300)
     o = model.statespace().output_labels
     rows = [o.index("sth_acc_z"), o.index("seat_pan_force_z"), o.index("seat_force_z")]
+    assert ev.modal_channels[rows, 0].all(), ev.channel_error[rows, 0]
     a = ev(f, rows, [0])
     b = ev.solve(f, rows, [0])
     assert np.max(np.abs(a - b) / np.abs(b)) < 1e-10
+    whole, direct = ev(f), ev.solve(f)
+    scale = np.max(np.abs(direct), axis=2, keepdims=True)
+    assert np.all(np.abs(whole - direct) <= 1e-10 * scale)
+
+
+def test_the_modal_check_is_per_channel():
+    """A channel that passes keeps the modal form when another fails: with rtol = 0 only
+    an exact channel passes (a pure feedthrough, zero C row), and a call that asks for a
+    failing channel is answered by the solve."""
+    a = np.array([[0.0, 1.0], [-400.0, -4.0]])
+    sys = control.ss(a, [[0.0], [1.0]], [[1.0, 0.0], [0.0, 0.0]], [[0.0], [0.5]])
+    ev = ModalEvaluator(sys, rtol=0.0)
+    assert ev.modal_channels[1, 0] and ev.channel_error[1, 0] == 0.0
+    assert ev.modal == bool(ev.modal_channels[0, 0])
+    f = np.linspace(0.1, 10, 40)
+    assert np.array_equal(ev(f, [1], [0]), np.full((1, 1, f.size), 0.5 + 0j))
+    s = 2j * np.pi * f
+    assert np.allclose(ev(f)[0, 0], 1.0 / (s**2 + 4 * s + 400), rtol=1e-12)
+    ok = ModalEvaluator(sys)
+    assert ok.modal and ok.modal_channels.all() and ok.modal_error <= 1e-10
 
 
 def test_freqresp_keeps_the_order_and_shape_of_the_frequencies():

@@ -45,7 +45,12 @@ class ModalEvaluator:
       lightly damped resonance, where an eigenvalue's rounding error
       ``eps ||A||`` is not small against ``|s - lambda|``.
 
-    On the shipped models the modal form is used and agrees with the solve to
+    The check is per channel (output, input): a channel whose output row sums
+    large terms that cancel (the surface acceleration of a stiff seat cushion,
+    whose row holds the node's stiffness over its damping) can fail it while
+    the others pass. A call takes the modal form when every channel it asks
+    for passes, and the solve otherwise. On the shipped models the modal form
+    serves the transmissibility, seat force and apparent-mass channels, to
     about 1e-12 of each channel's largest value.
 
     Parameters
@@ -54,6 +59,21 @@ class ModalEvaluator:
     rtol : float
         Accuracy asked of the modal form, relative to each channel's largest
         value at the check frequencies.
+
+    Attributes
+    ----------
+    modal : bool
+        Whether the modal form serves every channel.
+    modal_channels : numpy.ndarray
+        Boolean, shape (outputs, inputs): the channels the modal form serves.
+    channel_error : numpy.ndarray
+        Largest difference of the modal form from the solve at the check
+        frequencies, relative to each channel's largest value, shape
+        (outputs, inputs) (infinite where there is no modal form).
+    modal_error : float
+        The largest of ``channel_error``.
+    condition : float
+        Condition number of the eigenvector matrix.
 
     Examples
     --------
@@ -69,9 +89,8 @@ class ModalEvaluator:
         self.C = np.asarray(sys.C, dtype=float)
         self.D = np.asarray(sys.D, dtype=float)
         self.has_feedthrough = bool(np.any(self.D))
-        self.modal = False
         self.condition = 1.0
-        self.modal_error = np.inf
+        self.channel_error = np.full(self.D.shape, np.inf)
         if self.A.shape[0]:
             eigenvalues, vectors = np.linalg.eig(self.A)
             self.condition = float(np.linalg.cond(vectors))
@@ -81,8 +100,10 @@ class ModalEvaluator:
                 self.right = np.linalg.solve(vectors, self.B)     # (n, m)
                 # residues r_k = (C v_k)(w_k B), shape (p, m, n)
                 self.residues = self.left[:, None, :] * self.right.T[None, :, :]
-                self.modal_error = self._check_modal()
-                self.modal = self.modal_error <= rtol
+                self.channel_error = self._check_modal()
+        self.modal_channels = self.channel_error <= rtol
+        self.modal = bool(self.modal_channels.all()) and self.A.shape[0] > 0
+        self.modal_error = float(np.max(self.channel_error, initial=0.0))
         self.rtol = rtol
 
     def check_frequencies_hz(self) -> np.ndarray:
@@ -94,15 +115,16 @@ class ModalEvaluator:
         near = np.concatenate([at_modes * 0.998, at_modes * 1.002])
         return np.unique(np.concatenate([near, np.logspace(-2, 3, 11)]))
 
-    def _check_modal(self) -> float:
+    def _check_modal(self) -> np.ndarray:
+        """Relative error of the modal form per channel, shape (outputs, inputs)."""
         f = self.check_frequencies_hz()
         g = 1.0 / (2j * np.pi * f[:, None] - self.eigenvalues[None, :])
         modal = np.einsum("pn,fn,nm->pmf", self.left, g, self.right, optimize=True) + self.D[:, :, None]
         direct = self.solve(f)
         scale = np.max(np.abs(direct), axis=2)
         error = np.max(np.abs(modal - direct), axis=2)
-        live = scale > 0
-        return float(np.max(error[live] / scale[live])) if np.any(live) else 0.0
+        # a channel that is zero at every check frequency in the solve (no path from that input) passes
+        return np.divide(error, scale, out=np.zeros_like(error), where=scale > 0)
 
     def solve(self, frequency_hz: np.ndarray, outputs=None, inputs=None) -> np.ndarray:
         """Response by a batched linear solve, shape (outputs, inputs, frequencies)."""
@@ -124,11 +146,11 @@ class ModalEvaluator:
 
         ``outputs`` and ``inputs`` (index arrays) restrict the channels computed.
         """
-        if not self.modal:
-            return self.solve(frequency_hz, outputs, inputs)
-        f = np.ravel(frequency_hz)
         rows = slice(None) if outputs is None else np.atleast_1d(outputs)
         cols = slice(None) if inputs is None else np.atleast_1d(inputs)
+        if not self.modal_channels[rows][:, cols].all() or not self.A.shape[0]:
+            return self.solve(frequency_hz, outputs, inputs)
+        f = np.ravel(frequency_hz)
         g = np.subtract((2j * np.pi) * f[None, :], self.eigenvalues[:, None])
         np.reciprocal(g, out=g)                                           # (n, F)
         residues = self.residues[rows][:, cols]

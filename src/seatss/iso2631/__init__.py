@@ -17,6 +17,9 @@ assessment
 recording
     Recordings as loggers and spreadsheets write them (:func:`read_recording`): format,
     columns, units and time base found or stated, the samples read again in pieces.
+recording_format
+    How a recording's text is laid out: encoding, delimiter, decimal mark, header, and
+    which columns are the time and the accelerations.
 chunked
     The evaluation of a record in pieces, the filter states carried across.
 comfort_io
@@ -84,7 +87,7 @@ _NAMES = {
     "weighted_rms_from_psd": "seatss.iso2631.signals",
 }
 #: The modules, reachable as attributes.
-_MODULES = ("assessment", "chunked", "comfort_io", "digital", "recording", "signals", "weighting")
+_MODULES = ("assessment", "chunked", "comfort_io", "digital", "recording", "recording_format", "signals", "weighting")
 
 __all__ = [
     "WEIGHTINGS",

@@ -13,7 +13,8 @@ and the last line and an exact count of the data lines, a scan of the bytes), an
 returns a :class:`Recording` whose :meth:`~seatss.iso2631.Recording.chunks` parse and
 check the samples in pieces (m/s^2), so that memory does not grow with the record and
 the file is parsed once (a file of one piece is parsed, and checked, by
-:func:`read_recording` itself).
+:func:`read_recording` itself). The format and the columns are found by
+:mod:`seatss.iso2631.recording_format`.
 
 Format, found from the start of the file
 ----------------------------------------
@@ -73,13 +74,10 @@ Examples
 
 from __future__ import annotations
 
-import codecs
-import csv
 import importlib
 import io
 import math
 import queue
-import re
 import threading
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -87,7 +85,21 @@ from typing import Iterator, Mapping
 
 import numpy as np
 
-from seatss.iso2631.assessment import AXES, evaluation_constant
+from seatss.iso2631.assessment import evaluation_constant
+from seatss.iso2631.recording_format import (
+    ACCELERATION_UNITS,
+    DELIMITER_NAMES,
+    SNIFF_LINES,
+    TIME_UNITS,
+    Head,
+    Plan,
+    ascii_compatible,
+    parse_column_map,
+    plan_columns,
+    printed_resolution,
+    read_head,
+    split_fields,
+)
 from seatss.progress import Progress
 
 __all__ = [
@@ -99,26 +111,8 @@ __all__ = [
     "parse_column_map",
 ]
 
-#: Seconds per unit of a time column.
-TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6}
-#: Acceleration units of a column, with the m/s^2 of one (g: standard gravity).
-ACCELERATION_UNITS = ("m/s2", "g")
 #: Bytes read and parsed at once (memory per piece; a 3-axis CSV row is about 34 bytes).
 BLOCK_BYTES = 16 << 20
-#: Bytes at the start (and end) of a file read to find its format.
-_SNIFF_BYTES = 64 << 10
-#: Data lines looked at to find the delimiter, decimal mark and time resolution.
-_SNIFF_LINES = 200
-#: A header must start within this many bytes (comment lines before it included).
-_MAX_HEADER_BYTES = 1 << 20
-_DELIMITERS = ("\t", ";", ",", "|", " ")
-_DELIMITER_NAMES = {"\t": "tab", ";": "semicolon", ",": "comma", "|": "bar", " ": "spaces"}
-
-_TIME_NAME = re.compile(r"^(?:time|t|timestamp)(?:_(s|ms|us|µs|μs))?$")
-_AXIS_NAME = re.compile(r"^(?:a|acc|accel|acceleration)?_?([xyz])$")
-_BRACKETS = re.compile(r"^(.*?)\s*[\[(]\s*([^\])]*?)\s*[\])]\s*$")
-_NUMBER = re.compile(r"^[+-]?(\d*)(?:[.,](\d*))?(?:[eE]([+-]?\d+))?$")
-_DECIMAL_COMMA = re.compile(r"^[+-]?\d*,\d+(?:[eE][+-]?\d+)?$")
 
 
 def import_quietly(*modules: str) -> None:
@@ -131,369 +125,6 @@ def import_quietly(*modules: str) -> None:
             return
 
 
-def _standard_gravity() -> float:
-    return float(evaluation_constant("recording", "standard_gravity_m_s2"))
-
-
-# --------------------------------------------------------------------------- names and units
-
-def _split_name(cell: str) -> tuple[str, str | None]:
-    """``("time", "ms")`` for ``Time [ms]``; the base name lower-case with ``_`` separators."""
-    match = _BRACKETS.match(cell)
-    base, unit = (match.group(1), match.group(2)) if match else (cell, None)
-    return re.sub(r"[\s\-.]+", "_", base.strip().lower()).strip("_"), unit
-
-
-def _time_unit_of(cell: str) -> tuple[bool, str | None]:
-    """Whether a header cell names a time column, and the unit it states (or None)."""
-    base, bracket = _split_name(cell)
-    match = _TIME_NAME.match(base)
-    if not match:
-        return False, None
-    unit = match.group(1) or bracket
-    return True, None if unit is None else _normal_time_unit(unit, cell)
-
-
-def _normal_time_unit(unit: str, where: str) -> str:
-    text = unit.strip().lower().replace("µ", "u").replace("μ", "u")
-    text = {"sec": "s", "secs": "s", "seconds": "s", "msec": "ms", "usec": "us"}.get(text, text)
-    if text not in TIME_UNITS:
-        raise ValueError(f"time unit {unit!r} of {where!r}: expected one of {', '.join(TIME_UNITS)}")
-    return text
-
-
-def _axis_of(cell: str) -> tuple[str | None, str | None]:
-    """``("az", "g")`` for ``Z [g]``: the axis a header cell names (or None) and its stated unit."""
-    base, bracket = _split_name(cell)
-    match = _AXIS_NAME.match(base)
-    return (f"a{match.group(1)}" if match else None), bracket
-
-
-def _normal_acceleration_unit(unit: str, where: str) -> str:
-    text = unit.strip().lower().replace(" ", "").replace("²", "2").replace("^", "").replace("**", "")
-    text = text.replace("·", "*").replace("*", "")
-    if text in ("m/s2", "ms-2", "m/s/s"):
-        return "m/s2"
-    if text in ("g", "gn", "g0"):
-        return "g"
-    raise ValueError(f"unit {unit!r} of {where!r} is not an acceleration unit seatss reads "
-                     f"({', '.join(ACCELERATION_UNITS)})")
-
-
-def parse_column_map(text: str | Mapping[str, str] | None) -> dict[str, str]:
-    """``ax=COL,ay=COL,az=COL`` (``--columns``) as ``{axis: column}``.
-
-    Examples
-    --------
-    >>> parse_column_map("az=Acc Z [g], ax=X")
-    {'az': 'Acc Z [g]', 'ax': 'X'}
-    """
-    if text is None:
-        return {}
-    if isinstance(text, Mapping):
-        items = list(text.items())
-    else:
-        items = []
-        for part in text.split(","):
-            axis, sep, column = part.partition("=")
-            if not sep or not axis.strip() or not column.strip():
-                raise ValueError(f"--columns expects AXIS=COLUMN pairs separated by commas "
-                                 f"(ax=X,az=Z), got {text!r}")
-            items.append((axis, column))
-    out: dict[str, str] = {}
-    for axis, column in items:
-        axis = str(axis).strip().lower()
-        if axis not in AXES:
-            raise ValueError(f"--columns: {axis!r} is not an axis; axes are {', '.join(AXES)}")
-        if axis in out:
-            raise ValueError(f"--columns names {axis} twice")
-        out[axis] = str(column).strip()
-    return out
-
-
-# --------------------------------------------------------------------------- format
-
-def _encoding(path: Path, head: bytes) -> str:
-    if head.startswith((codecs.BOM_UTF32_LE, codecs.BOM_UTF32_BE)):
-        return "utf-32"
-    if head.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
-        return "utf-16"
-    if head.startswith(codecs.BOM_UTF8):
-        return "utf-8-sig"
-    if b"\x00" in head:
-        line = head[:head.index(b"\x00")].count(b"\n") + 1
-        raise ValueError(f"{path}, line {line}: NUL bytes: not a text file, or UTF-16 without a byte order "
-                         f"mark; save it as UTF-8 text")
-    try:
-        codecs.getincrementaldecoder("utf-8")().decode(head, final=False)
-        return "utf-8"
-    except UnicodeDecodeError:
-        pass
-    try:
-        head.decode("cp1252")
-        return "cp1252"
-    except UnicodeDecodeError as error:
-        line = head[:error.start].count(b"\n") + 1
-        raise ValueError(f"{path}, line {line}: byte {head[error.start:error.start + 1]!r} is neither UTF-8 nor "
-                         f"Windows-1252 text; save the file as UTF-8") from None
-
-
-def _ascii_compatible(encoding: str) -> bool:
-    return encoding in ("utf-8", "utf-8-sig", "cp1252")
-
-
-def _split(line: str, delimiter: str) -> list[str]:
-    if delimiter == " ":
-        return line.split()
-    return [cell.strip() for cell in next(csv.reader([line], delimiter=delimiter))]
-
-
-def _is_number(cell: str, decimal: str) -> bool:
-    text = cell.strip().strip('"')
-    if decimal == ",":
-        text = text.replace(",", ".")
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
-def _delimiter(header: str, sample: list[str]) -> str:
-    lines = [header, *sample]
-    for candidate in _DELIMITERS:
-        counts = {len(_split(line, candidate)) for line in lines}
-        if len(counts) == 1 and counts.pop() >= 2:
-            return candidate
-    return ","
-
-
-def _decimal(path: Path, delimiter: str, sample: list[str], first_line: int) -> str:
-    if delimiter == ",":
-        return "."
-    comma = dot = None
-    for number, line in enumerate(sample, start=first_line):
-        for cell in _split(line, delimiter):
-            text = cell.strip('"')
-            if _DECIMAL_COMMA.match(text) and comma is None:
-                comma = (number, text)
-            elif "." in text and _is_number(text, ".") and dot is None:
-                dot = (number, text)
-    if comma and dot:
-        raise ValueError(f"{path}, line {max(comma[0], dot[0])}: numbers with a decimal comma "
-                         f"({comma[1]!r}, line {comma[0]}) and with a decimal point ({dot[1]!r}, line {dot[0]})")
-    return "," if comma else "."
-
-
-def _resolution(cells: list[str]) -> float | None:
-    """The finest resolution printed among number cells (``0.001`` for ``1.234``)."""
-    finest = None
-    for cell in cells:
-        match = _NUMBER.match(cell.strip().strip('"'))
-        if not match:
-            continue
-        decimals = len(match.group(2) or "")
-        exponent = int(match.group(3) or 0)
-        step = 10.0 ** (exponent - decimals)
-        finest = step if finest is None else min(finest, step)
-    return finest
-
-
-@dataclass(frozen=True)
-class _Head:
-    encoding: str
-    comments: tuple[str, ...]
-    header_line: int          # 0: no header
-    header: tuple[str, ...]   # cells (numbers "1", "2", ... without a header)
-    data_line: int            # line of the first data line
-    data_offset: int          # bytes (ASCII-compatible encodings) or lines to skip (others)
-    sample: tuple[str, ...]
-    delimiter: str
-    decimal: str
-
-
-def _read_head(path: Path) -> _Head:
-    with open(path, "rb") as handle:
-        raw = handle.read(_SNIFF_BYTES)
-        at_end = len(raw) < _SNIFF_BYTES
-        encoding = _encoding(path, raw)
-        while not at_end and len(raw) < _MAX_HEADER_BYTES and raw.count(b"\n") <= _SNIFF_LINES + 50:
-            more = handle.read(_SNIFF_BYTES)
-            at_end = len(more) < _SNIFF_BYTES
-            raw += more
-    if _ascii_compatible(encoding):
-        text = raw.decode(encoding, errors="replace")
-        lines = text.split("\n")
-        raw_lines = raw.split(b"\n")
-    else:
-        text = raw.decode(encoding, errors="ignore")
-        lines = text.split("\n")
-        raw_lines = None
-    if "\r" in text and "\n" not in text:
-        raise ValueError(f"{path}: lines end in CR only (old Mac text); save the file with LF or CRLF line ends")
-    complete = lines if at_end else lines[:-1]
-    comments: list[str] = []
-    header_index = None
-    for index, line in enumerate(complete):
-        stripped = line.strip()
-        if not stripped:
-            continue
-        if stripped.startswith("#"):
-            comments.append(stripped.lstrip("#").strip())
-            continue
-        header_index = index
-        break
-    if header_index is None:
-        raise ValueError(f"{path}: no header line and no data (only comments or blank lines)")
-    header_text = complete[header_index].strip()
-    sample: list[str] = []
-    for line in complete[header_index + 1:]:
-        stripped = line.strip()
-        if stripped and not stripped.startswith("#"):
-            sample.append(stripped)
-        if len(sample) >= _SNIFF_LINES:
-            break
-    delimiter = _delimiter(header_text, sample)
-    cells = _split(header_text, delimiter)
-    decimal = _decimal(path, delimiter, [header_text, *sample], header_index + 1)
-    no_header = all(_is_number(cell, decimal) for cell in cells)
-    if no_header:
-        sample = [header_text, *sample][:_SNIFF_LINES]
-        data_index = header_index
-        header = tuple(str(i) for i in range(1, len(cells) + 1))
-        header_line = 0
-    else:
-        data_index = header_index + 1
-        header = tuple(cell.strip('"').strip() for cell in cells)
-        header_line = header_index + 1
-    if raw_lines is not None:
-        offset = sum(len(line) + 1 for line in raw_lines[:data_index])
-    else:
-        offset = data_index
-    return _Head(encoding, tuple(comments), header_line, header, data_index + 1, offset, tuple(sample),
-                 delimiter, decimal)
-
-
-# --------------------------------------------------------------------------- columns
-
-def _find_column(name: str, header: tuple[str, ...], what: str, path: Path, line: int) -> int:
-    if name in header:
-        return header.index(name)
-    lower = [cell.lower() for cell in header]
-    if lower.count(name.lower()) == 1:
-        return lower.index(name.lower())
-    if name.isdigit() and 1 <= int(name) <= len(header):
-        return int(name) - 1
-    raise ValueError(f"{path}, line {line}: {what}: no column {name!r}; columns: {', '.join(map(repr, header))}")
-
-
-@dataclass(frozen=True)
-class _Plan:
-    """Which columns are read, and how they become seconds and m/s^2."""
-
-    ncols: int
-    time_index: int | None
-    time_scale: float
-    axis_index: dict
-    axis_scale: dict
-
-
-def _plan(path: Path, head: _Head, time_column, time_unit, fs_hz, columns: dict, units) -> tuple:
-    header = head.header
-    line = head.header_line or head.data_line
-    if len(set(header)) != len(header):
-        repeated = sorted({c for c in header if header.count(c) > 1})
-        raise ValueError(f"{path}, line {line}: column {', '.join(map(repr, repeated))} appears twice")
-    empty = [i + 1 for i, cell in enumerate(header) if not cell]
-    if empty:
-        raise ValueError(f"{path}, line {line}: column {empty[0]} has no name")
-    if time_unit is not None:
-        time_unit = _normal_time_unit(time_unit, "--time-unit")
-    if units is not None and units not in ACCELERATION_UNITS:
-        raise ValueError(f"--units must be one of {', '.join(ACCELERATION_UNITS)}, got {units!r}")
-    if head.header_line == 0 and not columns:
-        raise ValueError(f"{path}, line {line}: the first line holds numbers, not column names; name the "
-                         f"columns by number (from 1): --columns az=2 with --time-column 1, or --fs HZ")
-
-    # the time column
-    time_index = None
-    stated_time_unit = None
-    if time_column is not None:
-        if fs_hz is not None:
-            raise ValueError("give either --time-column or --fs, not both")
-        time_index = _find_column(str(time_column), header, "--time-column", path, line)
-        stated_time_unit = _time_unit_of(header[time_index])[1] if head.header_line else None
-    else:
-        candidates = [i for i, cell in enumerate(header) if head.header_line and _time_unit_of(cell)[0]]
-        if fs_hz is not None:
-            if candidates and not columns:
-                raise ValueError(f"{path}, line {line}: the file has a time column {header[candidates[0]]!r}; "
-                                 f"--fs is for a file without one (or name the axes with --columns to leave it out)")
-        elif len(candidates) > 1:
-            raise ValueError(f"{path}, line {line}: several time columns "
-                             f"({', '.join(repr(header[i]) for i in candidates)}); name one with --time-column")
-        elif candidates:
-            time_index = candidates[0]
-            stated_time_unit = _time_unit_of(header[time_index])[1]
-        else:
-            raise ValueError(f"{path}, line {line}: no time column (time_s, time, t or timestamp, a unit in "
-                             f"brackets allowed); name it with --time-column, or give --fs HZ for a file "
-                             f"without one")
-    if time_index is not None and stated_time_unit and time_unit and stated_time_unit != time_unit:
-        raise ValueError(f"{path}, line {line}: column {header[time_index]!r} is in {stated_time_unit}, "
-                         f"but --time-unit says {time_unit}")
-    unit = stated_time_unit or time_unit
-
-    # the acceleration columns
-    axis_index: dict[str, int] = {}
-    if columns:
-        for axis, name in columns.items():
-            index = _find_column(name, header, f"--columns {axis}", path, line)
-            if index == time_index:
-                raise ValueError(f"--columns {axis}={name}: that is the time column")
-            if index in axis_index.values():
-                raise ValueError(f"--columns: column {header[index]!r} is given for two axes")
-            axis_index[axis] = index
-    else:
-        unknown = []
-        for index, cell in enumerate(header):
-            if index == time_index:
-                continue
-            axis, _ = _axis_of(cell)
-            if axis is None:
-                unknown.append(cell)
-            elif axis in axis_index:
-                raise ValueError(f"{path}, line {line}: columns {header[axis_index[axis]]!r} and {cell!r} are "
-                                 f"both {axis}; pick one with --columns")
-            else:
-                axis_index[axis] = index
-        if unknown:
-            raise ValueError(f"{path}, line {line}: unknown column {', '.join(map(repr, unknown))}; seatss reads a "
-                             f"time column and ax, ay, az (or x, y, z; a unit in brackets allowed); name the axes "
-                             f"with --columns to leave other columns out")
-        if not axis_index:
-            raise ValueError(f"{path}, line {line}: no acceleration column; expected any of {', '.join(AXES)} "
-                             f"(or x, y, z) besides the time column")
-    axis_index = {axis: axis_index[axis] for axis in AXES if axis in axis_index}
-    axis_units: dict[str, str] = {}
-    stated_all = True
-    for axis, index in axis_index.items():
-        _, bracket = _axis_of(header[index]) if head.header_line else (None, None)
-        stated = _normal_acceleration_unit(bracket, header[index]) if bracket else None
-        if stated and units and stated != units:
-            raise ValueError(f"{path}, line {line}: column {header[index]!r} is in {stated}, but --units says {units}")
-        axis_units[axis] = stated or units or "m/s2"
-        stated_all &= bool(stated or units)
-    used = set(axis_index.values()) | ({time_index} if time_index is not None else set())
-    ignored = tuple(cell for i, cell in enumerate(header) if i not in used)
-    gravity = _standard_gravity()
-    plan = _Plan(len(header), time_index, TIME_UNITS[unit or "s"],
-                 axis_index, {axis: gravity if u == "g" else 1.0 for axis, u in axis_units.items()})
-    columns_used = ({"time": header[time_index]} if time_index is not None else {})
-    columns_used.update({axis: header[index] for axis, index in axis_index.items()})
-    return plan, unit, axis_units, stated_all, ignored, columns_used
-
-
 # --------------------------------------------------------------------------- blocks
 
 @dataclass(frozen=True)
@@ -502,7 +133,7 @@ class _Block:
 
     data: bytes
     path: Path
-    head: _Head
+    head: Head
     offset: int           # byte offset in the file (ASCII-compatible encodings), else -1
     known_line: int = 0   # the file line it starts at, when known without counting
 
@@ -522,9 +153,9 @@ class _Block:
         return self.head.data_line + lines
 
 
-def _raw_blocks(path: Path, head: _Head, block_bytes: int) -> Iterator[_Block]:
+def _raw_blocks(path: Path, head: Head, block_bytes: int) -> Iterator[_Block]:
     """The data in blocks that end at a line end, as ASCII-compatible bytes."""
-    if _ascii_compatible(head.encoding):
+    if ascii_compatible(head.encoding):
         with open(path, "rb") as handle:
             handle.seek(head.data_offset)
             position = head.data_offset
@@ -579,7 +210,7 @@ def _last_lines(block: _Block) -> list[str]:
         text = raw.decode("latin-1").strip()
         if text and not text.startswith("#"):
             lines.append(text)
-            if len(lines) >= _SNIFF_LINES:
+            if len(lines) >= SNIFF_LINES:
                 break
     return lines[::-1]
 
@@ -594,7 +225,7 @@ def _line_of_row(block: _Block, row: int) -> int:
 class _Reader:
     """Parses blocks of a recording into arrays of the used columns (time first, then the axes)."""
 
-    def __init__(self, path: Path, head: _Head, plan: _Plan):
+    def __init__(self, path: Path, head: Head, plan: Plan):
         self.path = path
         self.head = head
         self.plan = plan
@@ -629,7 +260,7 @@ class _Reader:
         for row, (number, text) in enumerate(_data_lines(block)):
             if row < start_row:
                 continue
-            cells = _split(text, self.head.delimiter)
+            cells = split_fields(text, self.head.delimiter)
             if len(cells) != self.plan.ncols:
                 raise ValueError(f"{self.path}, line {number}: {len(cells)} values for {self.plan.ncols} columns")
             for name, index in zip(self.names, self.indices):
@@ -718,8 +349,8 @@ class Recording:
     fs_hz: float
     start_s: float
     block_bytes: int = field(default=BLOCK_BYTES, repr=False)
-    _head: _Head = field(default=None, repr=False, compare=False)
-    _plan: _Plan = field(default=None, repr=False, compare=False)
+    _head: Head = field(default=None, repr=False, compare=False)
+    _plan: Plan = field(default=None, repr=False, compare=False)
     _cached: list | None = field(default=None, repr=False, compare=False)
 
     @property
@@ -809,7 +440,7 @@ class Recording:
             "time_unit": self.time_unit,
             "time_resolution_s": self.time_resolution_s,
             "ignored_columns": list(self.ignored_columns),
-            "format": {"encoding": self.encoding, "delimiter": _DELIMITER_NAMES[self.delimiter],
+            "format": {"encoding": self.encoding, "delimiter": DELIMITER_NAMES[self.delimiter],
                        "decimal": self.decimal},
         }
 
@@ -819,7 +450,7 @@ _PIECES_AHEAD = 1
 _DONE = object()
 
 
-def _parsed_ahead(path: Path, head: _Head, plan: _Plan, block_bytes: int) -> Iterator[tuple[_Block, list]]:
+def _parsed_ahead(path: Path, head: Head, plan: Plan, block_bytes: int) -> Iterator[tuple[_Block, list]]:
     """``(block, parsed values)`` in order, parsed by a second thread a piece ahead of the caller.
 
     An error of the parser is raised here, in the caller's thread; when the caller stops
@@ -885,8 +516,8 @@ def _progress_bar(path: Path, label: str, progress: bool | None, block_bytes: in
     return Progress(max(1, size >> 20), f"{label} (MB)", enabled=progress)
 
 
-def _time_of(path: Path, line: str, number: int, head: _Head, plan: _Plan) -> float:
-    cells = _split(line, head.delimiter)
+def _time_of(path: Path, line: str, number: int, head: Head, plan: Plan) -> float:
+    cells = split_fields(line, head.delimiter)
     if len(cells) != plan.ncols:
         raise ValueError(f"{path}, line {number}: {len(cells)} values for {plan.ncols} columns")
     cell = cells[plan.time_index].strip('"')
@@ -943,8 +574,8 @@ def read_recording(path, time_column: str | None = None, time_unit: str | None =
         raise ValueError(f"--fs must be a positive sampling rate (Hz), got {fs_hz!r}")
     if not (isinstance(block_bytes, int) and block_bytes >= 1024):
         raise ValueError(f"block_bytes must be an integer of at least 1024, got {block_bytes!r}")
-    head = _read_head(path)
-    plan, unit, axis_units, stated_all, ignored, used = _plan(path, head, time_column, time_unit, fs_hz,
+    head = read_head(path)
+    plan, unit, axis_units, stated_all, ignored, used = plan_columns(path, head, time_column, time_unit, fs_hz,
                                                               parse_column_map(columns), units)
     # the parser's import (about 0.5 s) goes on in a second thread while the bytes are counted
     threading.Thread(target=import_quietly, args=("pandas",), name="seatss importing", daemon=True).start()
@@ -974,9 +605,9 @@ def read_recording(path, time_column: str | None = None, time_unit: str | None =
 
     resolution = 0.0
     if plan.time_index is not None:
-        cells = [_split(line, head.delimiter) for line in head.sample]
-        at_start = _resolution([c[plan.time_index] for c in cells if len(c) > plan.time_index])
-        at_end = _resolution([c[plan.time_index] for c in (_split(line, head.delimiter) for line in tail)
+        cells = [split_fields(line, head.delimiter) for line in head.sample]
+        at_start = printed_resolution([c[plan.time_index] for c in cells if len(c) > plan.time_index])
+        at_end = printed_resolution([c[plan.time_index] for c in (split_fields(line, head.delimiter) for line in tail)
                               if len(c) > plan.time_index])
         known = [r for r in (at_start, at_end) if r is not None]
         resolution = max(known) * plan.time_scale if known else 0.0
