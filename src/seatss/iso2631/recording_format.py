@@ -247,7 +247,7 @@ class Head:
 
 
 def read_head(path: Path) -> Head:
-    """The format of ``path`` from its first bytes (up to :data:`SNIFF_LINES` data lines)."""
+    """The format of ``path`` from its first bytes (up to ``SNIFF_LINES`` data lines)."""
     with open(path, "rb") as handle:
         raw = handle.read(_SNIFF_BYTES)
         at_end = len(raw) < _SNIFF_BYTES
