@@ -36,7 +36,7 @@ import seatss  # noqa: E402
 from seatss.analysis.diagnosis import diagnose  # noqa: E402
 from seatss.analysis.metrics import model_response  # noqa: E402
 from seatss.measured import MeasuredResponse  # noqa: E402
-from test_diagnosis import KINDS, base_model, effect_over_noise, hide, hypothesis_named, synthetic  # noqa: E402
+from test_diagnosis import KINDS, base_model, effect_over_noise, hide, hide_causes, synthetic  # noqa: E402
 
 SEEDS = (10, 11, 12)
 QUANTITY_KINDS = ("stiffness:kv2", "mass", "sensor-lowpass", "stiffness", "added-mode:pelvis")
@@ -120,20 +120,7 @@ def two_causes():
     for parameters in ("published", "calibrated"):
         model = base_model(parameters)
         for pair in PAIRS:
-            truth = model
-            for cause, value in pair:
-                p = truth.parameters
-                if cause.startswith("stiffness:"):
-                    symbol = cause.split(":")[1]
-                    truth = truth.with_parameters({symbol: p[symbol] * value})
-                elif cause == "mass":
-                    truth = truth.with_parameters({k: v * value for k, v in p.items() if k[0] in "mI" and k[1:].isdigit()})
-                elif cause == "sensor-delay":
-                    truth = truth.with_measurement(delay_s=value)
-                elif cause == "sensor-lowpass":
-                    truth = truth.with_measurement(lowpass_hz=value)
-                else:
-                    truth = hypothesis_named(model, cause).apply(truth, np.log(value), "2")
+            truth = hide_causes(model, pair)
             rng = np.random.default_rng(zlib.crc32(f"{pair}{parameters}".encode()))
             start = time.perf_counter()
             d = diagnose(model, synthetic(truth, rng, rng.uniform(0.01, 0.02), phase=True), progress=False)

@@ -149,14 +149,13 @@ TWO_CAUSES = {
 }
 
 
-@pytest.mark.parametrize("parameters", BASELINES)
-@pytest.mark.parametrize("case", sorted(TWO_CAUSES))
-def test_two_hidden_causes_are_both_found(case, parameters):
-    model = base_model(parameters)
+def hide_causes(model, causes):
+    """``model`` with every ``(cause, value)`` hidden: a stiffness or all masses scaled by the value,
+    a sensor's delay (s) or low-pass (Hz), or an added mode's (mass kg, frequency Hz, damping ratio)."""
     truth = model
-    for cause, value in TWO_CAUSES[case]:
+    for cause, value in causes:
         p = truth.parameters
-        if cause == "stiffness:kv2" or cause == "stiffness:kv5":
+        if cause.startswith("stiffness:"):
             symbol = cause.split(":")[1]
             truth = truth.with_parameters({symbol: p[symbol] * value})
         elif cause == "mass":
@@ -167,6 +166,14 @@ def test_two_hidden_causes_are_both_found(case, parameters):
             truth = truth.with_measurement(lowpass_hz=value)
         else:
             truth = hypothesis_named(model, cause).apply(truth, np.log(value), "2")
+    return truth
+
+
+@pytest.mark.parametrize("parameters", BASELINES)
+@pytest.mark.parametrize("case", sorted(TWO_CAUSES))
+def test_two_hidden_causes_are_both_found(case, parameters):
+    model = base_model(parameters)
+    truth = hide_causes(model, TWO_CAUSES[case])
     rng = np.random.default_rng(zlib.crc32(f"{case}{parameters}".encode()))
     diagnosis = diagnose(model, synthetic(truth, rng, 0.015, phase=True))
     found = [s.cause for s in diagnosis.steps]
