@@ -144,8 +144,16 @@ def test_stiff_cushions_converge_to_rigid_seat_in_a_full_model():
     b = freqresp(rigid, f)
     body = [i for i, n in enumerate(rigid.output_labels) if not n.endswith("_surface_acc_z")]
     assert np.max(np.abs(a[body] - b[body])) / np.max(np.abs(b[body])) < 1e-6
-    # The interface of a 1e12 N/m cushion with tissue damping alone is a node with a pole near
-    # ks / c = 4e9 rad/s: its acceleration, a difference of terms of that size, converges only to
-    # rounding (about 1e-2 here); test_ride checks the surface outputs of real cushions to 1e-9.
+    # The interface of a stiff cushion with tissue damping alone is a node with a pole near ks / c:
+    # its acceleration is a difference of terms of that size, so at 1e12 N/m it holds rounding
+    # (1e-2 to 1e-1, by machine). Below that, the surface converges to the rigid seat as 1/ks,
+    # like the body; test_ride checks the surface outputs of real cushions to 1e-9.
     surface = [i for i, n in enumerate(rigid.output_labels) if n.endswith("_surface_acc_z")]
-    assert surface and np.max(np.abs(a[surface] - b[surface])) < 5e-2
+    assert surface
+    gaps = []
+    for ks in (1e6, 1e7, 1e8, 1e9):
+        model = cushioned.with_parameters({**{n: ks for n in names}, **{n.replace("k", "c", 1): 0.0 for n in names}})
+        gaps.append(np.max(np.abs(freqresp(model.statespace(), f)[surface] - b[surface])))
+    ratios = np.array(gaps[:-1]) / np.array(gaps[1:])
+    assert np.all((ratios > 8) & (ratios < 12)), gaps          # one decade of ks, one decade of gap
+    assert gaps[-1] < 1e-4, gaps
