@@ -33,12 +33,11 @@ sys.path.insert(0, str(HERE.parent / "tests"))
 from reference_values import COMFORT_REFERENCE_RECORDS, PHONOMETRY_COMFORT, comfort_reference_record  # noqa: E402
 from seatss.cli import main  # noqa: E402
 from seatss.iso2631 import CrestFactorWarning, evaluate_axes  # noqa: E402
+from seatss.iso2631.assessment import evaluation_constant  # noqa: E402
 
 #: Sampling rate of the offset files (Hz) and their length (s).
 FS_HZ = 1000.0
 DURATION_S = 120.0
-#: Standard gravity (m/s^2), ISO 80000-3.
-G_M_S2 = 9.80665
 KEYS = ("a_w", "vdv", "mtvv", "msdv", "crest_factor")
 
 
@@ -56,19 +55,17 @@ def phonometry_agreement() -> dict:
                 warnings.simplefilter("ignore", CrestFactorWarning)   # the shock record: intended
                 ours = evaluate_axes(np.arange(n) / fs, axes, settled=settled)
             ref = PHONOMETRY_COMFORT[name]
-            pairs = [(f"{axis} {key}", values[key], ref[axis][key])
-                     for axis, values in ours["axes"].items() for key in KEYS]
+            pairs = [(key, values[key], ref[axis][key]) for axis, values in ours["axes"].items() for key in KEYS]
             if "a_v" in ref:
                 pairs += [("a_v", ours["a_v"], ref["a_v"]), ("a8", ours["health"]["a8"], ref["a8"])]
-            for label, value, reference in pairs:
-                key = label.split()[-1]
-                error = abs(value / reference - 1)
+            for key, value, reference in pairs:
                 if not settled and key == "msdv":
-                    label = f"{name} ({n / fs:.0f} s)"
-                    msdv_start[label] = max(msdv_start.get(label, 0.0), error)
-                    continue
-                bucket = start_up if (not settled and name == "sine" and key in ("mtvv", "crest_factor")) else worst
-                bucket[key] = max(bucket.get(key, 0.0), error)
+                    bucket, key = msdv_start, f"{name} ({n / fs:.0f} s)"
+                elif not settled and name == "sine" and key in ("mtvv", "crest_factor"):
+                    bucket = start_up
+                else:
+                    bucket = worst
+                bucket[key] = max(bucket.get(key, 0.0), abs(value / reference - 1))
         out["settled" if settled else "from rest"] = {
             "largest relative difference": {k: float(f"{v:.3g}") for k, v in worst.items()},
             **({"steady sine, start-up overshoot": {k: float(f"{v:.3g}") for k, v in start_up.items()},
@@ -95,8 +92,9 @@ def offset_agreement() -> dict:
     """The same noise with and without offsets, through the command line."""
     n = int(DURATION_S * FS_HZ)
     t = np.arange(n) / FS_HZ
-    cases = {"+1 g (m/s^2)": (G_M_S2, 1.0, "time_s,az"), "-1 g (m/s^2)": (-G_M_S2, 1.0, "time_s,az"),
-             "+1 g (column in g)": (G_M_S2, G_M_S2, "time_s,az [g]")}
+    g = float(evaluation_constant("recording", "standard_gravity_m_s2"))       # the g the reader uses
+    cases = {"+1 g (m/s^2)": (g, 1.0, "time_s,az"), "-1 g (m/s^2)": (-g, 1.0, "time_s,az"),
+             "+1 g (column in g)": (g, g, "time_s,az [g]")}
     out = {}
     with tempfile.TemporaryDirectory() as folder:
         for seed in (1, 2, 3):

@@ -98,6 +98,12 @@ def rank_of(diagnosis, cause):
     return None, None
 
 
+def _causes_explain(n: int) -> str:
+    """``"two physical causes explain"`` for n = 2."""
+    count = {1: "one", 2: "two", 3: "three"}.get(n, str(n))
+    return f"{count} physical cause explains" if n == 1 else f"{count} physical causes explain"
+
+
 def verdicts(results) -> list[str]:
     lines = ["## What the data can and cannot tell", ""]
     for title, _name, _posture, which, dataset in CASES[:4]:
@@ -121,16 +127,13 @@ def verdicts(results) -> list[str]:
         " share the load (k1 and the thigh) competes with the backrest, and apparent mass alone cannot fully"
         " separate them. The static check refuses any cause that moves the static apparent mass away from the"
         " measured 0.25 Hz value.")
-    NUMBER_WORDS = {1: 'one', 2: 'two', 3: 'three'}
     for title, _name, _posture, _which, dataset in CASES[4:]:
         d = results[title][0]
         steps = ", then ".join(f"`{s.cause}`" for s in d.steps) or "nothing"
         gain = d.steps[-1].gain_percent if d.steps else 0.0
         lines.append(f"- **{title}.** Accepted: {steps}; cumulative held-out gain {gain:.0f} %. A model this far off"
-                     " needs several changes at once (the calibration changes many); "
-                     f"{NUMBER_WORDS.get(len(d.steps), str(len(d.steps)))} physical cause{'s' if len(d.steps) != 1 else ''}"
-                     f" explain{'' if len(d.steps) != 1 else 's'} part of the discrepancy, and the order of the later"
-                     " ones is weak evidence.")
+                     f" needs several changes at once (the calibration changes many); {_causes_explain(len(d.steps))}"
+                     " part of the discrepancy, and the order of the later ones is weak evidence.")
     lines.append(
         "- **Limits.** Modulus-only data cannot tell a delay (invisible without phase), and where only the"
         " transmissibility is measured a mass change and a change of all stiffnesses look alike. The noise levels"

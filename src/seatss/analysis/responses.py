@@ -102,7 +102,7 @@ class ModalEvaluator:
                 self.residues = self.left[:, None, :] * self.right.T[None, :, :]
                 self.channel_error = self._check_modal()
         self.modal_channels = self.channel_error <= rtol
-        self.modal = bool(self.modal_channels.all()) and self.A.shape[0] > 0
+        self.modal = bool(self.modal_channels.all())
         self.modal_error = float(np.max(self.channel_error, initial=0.0))
         self.rtol = rtol
 
